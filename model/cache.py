@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import threading
 from collections import OrderedDict
+from concurrent.futures import Future
 from typing import NamedTuple
 
 __all__ = ["CacheInfo", "StageCache"]
@@ -28,13 +29,16 @@ class StageCache:
 
     ``cache(*key)`` returns the stored result for ``key`` or computes ``func(*key)``, stores it and
     drops the least recently used entry beyond ``maxsize``; ``info()`` (hits, misses, bound, size) and
-    ``clear()`` make it inspectable. Thread-safe for lookups (two threads asking for the same missing
-    key may both compute it; the results are equal)."""
+    ``clear()`` make it inspectable. Thread-safe, and a key is computed once: a thread asking for a key
+    another thread is computing waits for that result (counted as a hit) instead of computing it again
+    (the dashboard's map and point phases start together and share their first stages); an exception
+    of the computation reaches every waiting thread."""
 
     def __init__(self, name: str, func, maxsize: int, doc: str = ""):
         self.name, self.func, self.maxsize, self.doc = name, func, int(maxsize), doc
         self._data: OrderedDict = OrderedDict()
         self._lock = threading.Lock()
+        self._running: dict = {}  # key -> Future of the computation in progress
         self._hits = self._misses = 0
 
     def __call__(self, *key):
@@ -43,13 +47,30 @@ class StageCache:
                 self._hits += 1
                 self._data.move_to_end(key)
                 return self._data[key]
-            self._misses += 1
-        value = self.func(*key)
+            running = self._running.get(key)
+            if running is None:
+                self._misses += 1
+                running = self._running[key] = Future()
+                owner = True
+            else:
+                self._hits += 1
+                owner = False
+        if not owner:
+            return running.result()
+        try:
+            value = self.func(*key)
+        except BaseException as exc:
+            with self._lock:
+                del self._running[key]
+            running.set_exception(exc)
+            raise
         with self._lock:
+            del self._running[key]
             self._data[key] = value
             self._data.move_to_end(key)
             while len(self._data) > self.maxsize:
                 self._data.popitem(last=False)
+        running.set_result(value)
         return value
 
     def info(self) -> CacheInfo:
