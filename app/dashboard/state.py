@@ -33,8 +33,10 @@ from __future__ import annotations
 import asyncio
 import math
 import os
+import threading
 import time
 import traceback
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, fields, replace
 from functools import partial
 
@@ -452,6 +454,28 @@ def _check_job(job: Job) -> tuple:
 
 
 #: Time stamps of each phase: (computed, shown).
+#: Niceness added to the threads computing the point histories alongside the preview and the map (Linux
+#: schedules threads one by one): on the 2 shared cores the contours, which the user waits for first,
+#: take precedence over the histories when both want the same core.
+BACKGROUND_NICENESS = 10
+
+
+def _background_priority() -> None:
+    """Lower the scheduling priority of the calling thread by :data:`BACKGROUND_NICENESS` (Linux: a
+    thread's own niceness; elsewhere, or where it fails, nothing changes)."""
+    try:
+        tid = threading.get_native_id()
+        os.setpriority(os.PRIO_PROCESS, tid, os.getpriority(os.PRIO_PROCESS, tid) + BACKGROUND_NICENESS)
+    except (AttributeError, OSError):
+        pass
+
+
+#: The threads of the point histories computed alongside the map (two: an older request's histories,
+#: which go to the cache, do not hold up a newer request's).
+_POINTS_EXECUTOR = ThreadPoolExecutor(max_workers=2, thread_name_prefix="hushkit-points",
+                                      initializer=_background_priority)
+
+
 STAMPS = {0: ("preview_done", "preview_shown"), 1: ("map_done", "map_shown"), 2: ("points_done", "points_shown")}
 
 
@@ -720,23 +744,25 @@ class DashboardState(param.Parameterized):
     async def _work(self, gen: int, job: Job, first: asyncio.Future) -> None:
         """The session's worker: the phases of a request (the first already running as ``first``), each
         shown in order, the rest of a request skipped once a newer one is pending; then the pending
-        request, if any (off the event loop). After a preview (which leaves the request's trajectory,
-        engine state, sources and propagation chain in the model's caches) the point histories are
-        computed alongside the map's grid, on the second core (a newer request does not stop that
+        request, if any (off the event loop). With a preview, the point histories are computed alongside
+        the preview and the map's grid, in a second thread that shares the request's trajectory, engine
+        state and sources with them through the model's stage caches (a newer request does not stop that
         thread: its result goes to the cache); otherwise the phases run one after the other."""
         try:
             while True:
                 phases = self._phases(job)
-                early = None  # the point phase, running alongside the map phase
+                early = None  # the point phase, running alongside the preview and the map phase
+                if phases[0][0] == 0 and self._prefetch_points is not None:
+                    # the point histories need the trajectory, engine state and sources the preview
+                    # computes first (the model's stage caches compute each once and make the other
+                    # thread wait), not the grid's source sums and preparation: from then on they run on
+                    # the second core, at a lower priority than the contours
+                    early = asyncio.get_running_loop().run_in_executor(_POINTS_EXECUTOR, self._safe,
+                                                                   self._prefetch_points, job)
                 for i, (phase, fn) in enumerate(phases):
                     if i == 0:
                         out = await first
                     else:
-                        if phase == 1 and phases[0][0] == 0 and self._prefetch_points is not None:
-                            # the preview computed the trajectory, engine state, sources and chain: the
-                            # map's grid and the point histories now share only those cached stages
-                            early = asyncio.ensure_future(asyncio.to_thread(self._safe, self._prefetch_points,
-                                                                            job))
                         if phase == 2 and early is not None:
                             await early  # then compute_snapshot joins the two cached phases
                         out = await asyncio.to_thread(self._safe, fn, job)

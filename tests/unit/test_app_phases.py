@@ -341,3 +341,60 @@ def test_preview_is_shown_first_and_never_current(real):
     # 3.1: preview, its blocked full map; then 3.2 (pending): preview, full map; 3.1's points never ran
     assert grids[2:] == [(3.1, PREVIEW), (3.1, SPACING), (3.2, PREVIEW), (3.2, SPACING)]
     assert st.snapshot.complete and _glide(st.snapshot.job) == 3.2 and not st.preview
+
+
+def test_point_histories_start_with_the_preview_at_a_lower_priority(monkeypatch):
+    """With a preview (served), the default phases start the point histories together with the preview:
+    they share its trajectory, engine state and sources (computed once, the model's stage caches) and run
+    at a lower scheduling priority (Linux: the thread's own niceness), so the contours come first. The
+    shown snapshot is the one the phases give in order."""
+    import os
+
+    import app.dashboard.state as state_mod
+
+    events, lock = [], threading.Lock()
+
+    def log(what, job):
+        with lock:
+            events.append((what, job.grid_spacing, time.perf_counter()))
+
+    real_map, real_points = state_mod.compute_map_snapshot, state_mod.compute_points
+    nice = {}
+
+    def cmap(job):
+        log("map start", job)
+        try:
+            return real_map(job)
+        finally:
+            log("map end", job)
+
+    def cpoints(job):
+        log("points start", job)
+        if hasattr(os, "getpriority"):
+            nice["points"] = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+        return real_points(job)
+
+    monkeypatch.setattr(state_mod, "compute_map_snapshot", cmap)
+    monkeypatch.setattr(state_mod, "compute_points", cpoints)
+    job = Job(grid_spacing=SPACING, parameters=(("glide_slope", 3.35),))
+
+    async def run():
+        st = DashboardState(autostart=False, grid_spacing=SPACING, preview_spacing=PREVIEW)
+        st.set_value("glide_slope", 3.35)
+        t0 = time.perf_counter()
+        while (st.busy or st.points_busy) and time.perf_counter() - t0 < 60:
+            await asyncio.sleep(0.02)
+        return st
+
+    st = _run_async(run)
+    t = {(w, g): v for w, g, v in events}
+    assert ("points start", SPACING) in t
+    # started before the preview had finished (alongside it), not after the map phase
+    assert t[("points start", SPACING)] < t[("map end", PREVIEW)]
+    if hasattr(os, "getpriority") and "points" in nice:
+        assert nice["points"] >= os.getpriority(os.PRIO_PROCESS, 0) + state_mod.BACKGROUND_NICENESS or \
+            nice["points"] == 19  # the niceness saturates at 19
+    assert st.snapshot.complete and st.snapshot.job == st.job() and _glide(st.snapshot.job) == 3.35
+    ref = compute_snapshot(job)
+    assert st.snapshot.result.epnl == ref.result.epnl
+    assert np.array_equal(st.snapshot.z, ref.z)
