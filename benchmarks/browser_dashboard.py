@@ -4,11 +4,13 @@
 * **server start**: from the start of the process to ``/liveness`` answering (the warm-up computes the
   default scenario meanwhile) and the server's resident memory then;
 * **first page**: from ``page.goto`` to the status line reading *current* (every panel of the default
-  design drawn), on the freshly started server;
+  design drawn; the page's own record of it and the second animation frame after it), on the freshly
+  started server;
 * **slider moves**: ``--moves`` key presses on the threshold-crossing-height slider (+1 ft each, new model
   inputs every time): the time from the key press to the first and to the last change of the map's
   filled-contour data in the browser, to the second animation frame after the last one (the redrawn
-  canvas), to the status "map current" and to every panel current; medians over the moves;
+  canvas), to the status "map current" and to every panel current (the page's own records of the
+  status line and the second animation frame after them, ``tests/browser/probes.py``); medians;
 * **memory**: resident memory of the server with ``--sessions`` more sessions open that computed other
   procedures, and after every session closed (the server drops its cached results when the last session
   closes, ``app.dashboard.app.on_session_destroyed``, then warms the default scenario again).
@@ -35,7 +37,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from tests.browser.probes import CHROMIUM_ARGS, PAINT_HOOK  # noqa: E402  (shared with the browser tests)
+from tests.browser.probes import CHROMIUM_ARGS, PAINT_HOOK, STATE_HOOK, wait_state  # noqa: E402  (shared with the browser tests)
 
 ARTIFACTS = ROOT / "tests" / "artifacts"
 TIMEOUT_MS = 180_000
@@ -47,6 +49,29 @@ def _rss_mb(pid: int) -> float:
         if line.startswith("VmRSS:"):
             return float(line.split()[1]) / 1024.0
     return float("nan")
+
+
+def _cpu_s(pid: int) -> float:
+    """CPU time [s] (user + system, every thread) process ``pid`` has used (/proc/PID/stat)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _chromium_cpu_s() -> float:
+    """CPU time [s] used by every running Chromium process (the browser, renderers, GPU and utility
+    processes) of this machine."""
+    total = 0.0
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                if b"chromium" in (d / "cmdline").read_bytes().split(b"\0")[0]:
+                    total += _cpu_s(int(d.name))
+            except OSError:
+                pass
+    return total
 
 
 def _free_port() -> int:
@@ -92,19 +117,20 @@ def slider_moves(page, n: int) -> dict:
         t0 = time.time() * 1000.0
         page.keyboard.press("ArrowRight")
         page.wait_for_function("() => window.__hk.paint.length > 0", polling=50, timeout=TIMEOUT_MS)
-        page.locator("#hk-map-state").filter(has_text="current").wait_for(timeout=TIMEOUT_MS)
-        t_map = time.time() * 1000.0
-        _wait_current(page)
-        t_all = time.time() * 1000.0
+        # the page's own records of the status line (STATE_HOOK): when it said so, and was repainted
+        s_map = wait_state(page, t0, "map", TIMEOUT_MS)
+        s_all = wait_state(page, t0, "all", TIMEOUT_MS)
         page.wait_for_timeout(500)
         hk = page.evaluate("() => window.__hk")
         moves.append({"first_patch": hk["patch"][0] - t0 if hk["patch"] else None,
+                      "first_paint": hk["paint"][0] - t0 if hk["paint"] else None,
                       "last_patch": hk["patch"][-1] - t0 if hk["patch"] else None,
                       "last_paint": hk["paint"][-1] - t0 if hk["paint"] else None,
-                      "patches": len(hk["patch"]), "map_current_seen": t_map - t0, "all_current_seen": t_all - t0})
+                      "patches": len(hk["patch"]), "map_current": s_map["t_paint"] - t0,
+                      "all_current": s_all["t_paint"] - t0})
     return {"moves": n, "median_s": {k: _median(m[k] for m in moves) for k in
-                                     ("first_patch", "last_patch", "last_paint", "map_current_seen",
-                                      "all_current_seen")},
+                                     ("first_patch", "first_paint", "last_patch", "last_paint", "map_current",
+                                      "all_current")},
             "patches_per_move": statistics.median(m["patches"] for m in moves), "raw_ms": moves}
 
 
@@ -150,15 +176,16 @@ def main() -> None:
             browser = p.chromium.launch(executable_path=chromium, headless=True, args=CHROMIUM_ARGS)
             blocked: list = []
             ctx = browser.new_context(viewport={"width": 1400, "height": 900})
+            ctx.add_init_script(f"({STATE_HOOK})()")  # the status line's states, recorded by the page
             page = ctx.new_page()
             _guard(page, blocked)
             t0 = time.time()
             page.goto(base + "/main", timeout=TIMEOUT_MS, wait_until="commit")
             res["first_page_response_s"] = round(time.time() - t0, 2)  # the server built the session's page
             page.locator(".bk-Figure").first.wait_for(timeout=TIMEOUT_MS)
-            res["first_page_map_figure_s"] = round(time.time() - t0, 2)
-            _wait_current(page)
-            res["first_page_current_s"] = round(time.time() - t0, 2)
+            res["first_page_map_figure_seen_s"] = round(time.time() - t0, 2)  # Playwright's polling included
+            first = wait_state(page, 1000.0 * t0, "all", TIMEOUT_MS)
+            res["first_page_current_s"] = round(first["t_paint"] / 1000.0 - t0, 2)  # said and repainted
             page.wait_for_timeout(500)
             ctx2 = browser.new_context(viewport={"width": 1400, "height": 900})
             page2 = ctx2.new_page()
@@ -169,7 +196,13 @@ def main() -> None:
             res["second_page_current_s"] = round(time.time() - t0, 2)
             ctx2.close()
             if args.moves:
+                cpu0 = _cpu_s(proc.pid), _chromium_cpu_s(), time.time()
                 res["slider"] = slider_moves(page, args.moves)
+                cpu1 = _cpu_s(proc.pid), _chromium_cpu_s(), time.time()
+                # per move, including the 0.5 s pause after each move's last update (an idle page)
+                res["slider"]["cpu_per_move_s"] = {"server": round((cpu1[0] - cpu0[0]) / args.moves, 3),
+                                                   "chromium": round((cpu1[1] - cpu0[1]) / args.moves, 3),
+                                                   "wall": round((cpu1[2] - cpu0[2]) / args.moves, 3)}
                 res["load_average_after_moves"] = _load()
             others = []
             for i, name in zip(range(args.sessions), ("Steep approach", "Conventional approach", "LDLP approach")):
@@ -208,7 +241,8 @@ def main() -> None:
     res["load_average_end"] = _load()
     Path(args.out).write_text(json.dumps(res, indent=1))
     print(json.dumps({k: v for k, v in res.items() if k != "slider"} | (
-        {"slider_median_s": res["slider"]["median_s"]} if "slider" in res else {})))
+        {"slider_median_s": res["slider"]["median_s"], "cpu_per_move_s": res["slider"]["cpu_per_move_s"]}
+        if "slider" in res else {})))
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ from model.procedures import PROCEDURES
 from model.scenario import DEFAULT_GRID
 
 from .conftest import COMPUTE_TIMEOUT_MS, GRID_SPACING, ROOT, Tab
-from .probes import PAINT_HOOK
+from .probes import PAINT_HOOK, STATE_HOOK, wait_state
 
 APPROACHES = [n for n, p in PROCEDURES.items() if p.kind == "approach"]
 
@@ -88,6 +88,7 @@ def test_slider_changes_contours_and_metrics(tab, artifacts):
     server's own time stamps of each step (tests/artifacts/latency.json, docs/DASHBOARD.md)."""
     page = tab.page
     assert page.evaluate(PAINT_HOOK), "the map's contour source was not found in the page"
+    page.evaluate(STATE_HOOK)  # the page records the status line's states (found within 50 ms)
     page.wait_for_timeout(1000)  # let the first render of the page settle (measure the slider, not the load)
     # four moves to new model inputs (+0.1 deg each, 3.0 -> 3.4 deg); then back and forth over cached
     # inputs. HUSHKIT_LATENCY_MOVES=N (docs/DASHBOARD.md) makes N new-input moves of the threshold
@@ -112,10 +113,10 @@ def test_slider_changes_contours_and_metrics(tab, artifacts):
         epnl_then = tab.text("#hk-epnl")
         points_then = tab.text("#hk-points-state")
         _wait_text_change(tab, "#hk-area", area0)
-        page.locator("#hk-map-state").filter(has_text="current").wait_for(timeout=COMPUTE_TIMEOUT_MS)
-        t_map = time.time() * 1000.0
+        # when the page said "map current" and "current" (its own records, repainted), not when a poll saw it
+        t_map = wait_state(page, t0, "map", COMPUTE_TIMEOUT_MS)["t_paint"]
+        t_all = wait_state(page, t0, "all", COMPUTE_TIMEOUT_MS)["t_paint"]
         tab.wait_current()
-        t_all = time.time() * 1000.0
         page.wait_for_timeout(500)
         hk = page.evaluate("() => window.__hk")
         server = _server_times(tab)
@@ -126,7 +127,7 @@ def test_slider_changes_contours_and_metrics(tab, artifacts):
                       "contours_painted_ms": round(hk["paint"][0] - t0, 1) if hk["paint"] else None,
                       # with a preview, the first drawing is the coarse grid's and the last the full grid's
                       "full_contours_painted_ms": round(hk["paint"][-1] - t0, 1) if hk["paint"] else None,
-                      "map_current_seen_ms": round(t_map - t0, 1), "all_current_seen_ms": round(t_all - t0, 1),
+                      "map_current_ms": round(t_map - t0, 1), "all_current_ms": round(t_all - t0, 1),
                       "server_ms_after_keypress": rel, "server_apply_ms": server.get("apply_ms"),
                       "model_map_phase_ms": server.get("model_map_phase")})
         assert tab.text("#hk-epnl") != epnl0 or tab.text("#hk-area") != area0
@@ -149,10 +150,10 @@ def test_slider_changes_contours_and_metrics(tab, artifacts):
               "moves": moves,
               "median_s": med("contours_painted_ms", False),
               "median_new_inputs": {k: med(k, False) for k in ("contours_patched_ms", "contours_painted_ms",
-                                                              "full_contours_painted_ms", "map_current_seen_ms",
-                                                              "all_current_seen_ms")},
+                                                              "full_contours_painted_ms", "map_current_ms",
+                                                              "all_current_ms")},
               "median_cached_inputs": {k: med(k, True) for k in ("contours_patched_ms", "contours_painted_ms",
-                                                                "map_current_seen_ms", "all_current_seen_ms")}}
+                                                                "map_current_ms", "all_current_ms")}}
     try:
         result["load_average"] = list(os.getloadavg())
     except OSError:
@@ -160,7 +161,7 @@ def test_slider_changes_contours_and_metrics(tab, artifacts):
     (artifacts / "latency.json").write_text(json.dumps(result, indent=1))
     nw, ca = result["median_new_inputs"], result["median_cached_inputs"]
     print(f"\nslider -> redrawn contours (new inputs): median {nw['contours_painted_ms']} s, all panels "
-          f"{nw['all_current_seen_ms']} s; cached inputs {ca['contours_painted_ms']} s / {ca['all_current_seen_ms']} s "
+          f"{nw['all_current_ms']} s; cached inputs {ca['contours_painted_ms']} s / {ca['all_current_ms']} s "
           f"at grid {result['grid_spacing_m']:g} m")
     tab.assert_clean()
 
