@@ -7,7 +7,8 @@ tests, the ``hushkit report`` command). Rules (docs/DASHBOARD.md):
 
 * **newest request wins**: every job carries a generation number; a result whose generation is not the
   newest is cached but never shown; while a job runs, newer requests are coalesced into one pending job;
-* **cache**: :func:`compute_map_snapshot` and :func:`compute_snapshot` keep the last results by job
+* **cache**: :func:`compute_map_snapshot`, :func:`compute_view_snapshot` and :func:`compute_snapshot` keep
+  the last results by job
   (``pn.cache``; ``model.scenario`` caches the trajectory, engine state and sources by their own inputs);
 * **errors**: an ``InputError`` or any model exception becomes ``error`` (a message for the UI); the last
   good ``snapshot`` stays;
@@ -15,12 +16,14 @@ tests, the ``hushkit report`` command). Rules (docs/DASHBOARD.md):
   the newest request; ``points_busy`` is True while the histories at the observers are still computing.
 * **two phases**: a request first computes the map phase (:func:`compute_map_snapshot`: grid metric,
   contour areas, trajectory and emissions, no point histories; ``Snapshot.complete`` False), shows it,
-  then the point phase (:func:`compute_snapshot`: histories and spectra at the named points and the
-  selected observer, EPNL; ``complete`` True). A newer request skips the point phase of an older one.
+  then the point phase (:func:`compute_view_snapshot`: histories and spectra at the approach reference
+  point and the selected observer, EPNL; ``complete`` True; with a baseline pinned, :func:`compute_snapshot`
+  adds every named point, which the comparison table lists). A newer request skips the point phase of an
+  older one.
 * **preview**: with ``preview_spacing`` set (served sessions), the map phase on that coarser grid is
   computed and shown first (``preview`` True, ``busy`` still True: never current); its stages are then
-  cached, and the point histories (:func:`compute_points`) are computed alongside the map phase, in a
-  second thread; the map is still shown first.
+  cached, and the point histories (:func:`compute_points`) are computed alongside the preview and the map
+  phase, in a second thread of lower priority; the map is still shown first.
 
 A :class:`Snapshot` is everything the views draw: the model ``Result``, the gridded metric, contour areas,
 the selected observer's histories and the tables of :mod:`app.dashboard.tables`. ``DashboardState.timing``
@@ -69,6 +72,7 @@ __all__ = [
     "clear_cache",
     "compute_map_snapshot",
     "compute_snapshot",
+    "compute_view_snapshot",
     "default_grid_spacing",
     "default_preview_spacing",
     "release_memory",
@@ -262,6 +266,10 @@ class Snapshot:
     complete: bool = True
     #: levels whose contours reach the grid edge: their areas are lower bounds
     cut_levels: tuple = ()
+    #: True: ``result.points`` holds every named point (the approach reference point and the airport's
+    #: named points, as ``hushkit evaluate`` computes them; the exports and the baseline comparison);
+    #: False: the approach reference point only (what the panels show, :func:`compute_view_snapshot`)
+    named_points: bool = True
 
     def area_text(self, level: float, digits: int = 2) -> str:
         """The area above ``level`` [km²] as text, "≥ …" when the contour is cut by the grid edge."""
@@ -286,27 +294,23 @@ def _points_observer(points, i: int, note: str) -> ObserverData:
 
 
 def observer_data(result, x: float, y: float) -> ObserverData:
+    """Histories at runway-frame (x, y) on the ground (:func:`observer_at` of the result's points and
+    scenario)."""
+    return observer_at(result.points, result.scenario, x, y)
+
+
+def observer_at(points, scenario, x: float, y: float) -> ObserverData:
     """Histories at runway-frame (x, y) on the ground.
 
-    A named point of ``result.points`` within 1 m is reused (``evaluate`` computed it with
-    ``point_histories``); otherwise ``model.scenario.point_histories`` is called for the point (if the
-    model lacks it, the nearest named point is used and the note says so).
+    A point of ``points`` (a ``PointResult`` or None) within 1 m is reused; otherwise
+    ``model.scenario.point_histories`` computes the point for ``scenario``.
     """
-    pts = result.points
-    if pts is not None:  # a named point (e.g. the default, the approach reference point): already computed
-        d = np.hypot(pts.observers.x - x, pts.observers.y - y)
+    if points is not None:  # e.g. the default observer, the approach reference point: already computed
+        d = np.hypot(points.observers.x - x, points.observers.y - y)
         if d.min() < 1.0:
-            return _points_observer(pts, int(np.argmin(d)), "")
-    fn = getattr(msc, "point_histories", None)
-    if fn is not None:
-        obs = Observers.points(np.array([float(x)]), np.array([float(y)]), names=("selected",))
-        pts = fn(result.scenario, obs)
-        return _points_observer(pts, 0, "")
-    pts = result.points
-    d = np.hypot(pts.observers.x - x, pts.observers.y - y)
-    i = int(np.argmin(d))
-    return _points_observer(pts, i, f"nearest named point {pts.names[i]} ({d[i] / 1000:.1f} km from the "
-                                    "selected point; arbitrary observers need model.scenario.point_histories)")
+            return _points_observer(points, int(np.argmin(d)), "")
+    obs = Observers.points(np.array([float(x)]), np.array([float(y)]), names=("selected",))
+    return _points_observer(msc.point_histories(scenario, obs), 0, "")
 
 
 #: Snapshots kept by the dashboard's caches (each phase; least recently used dropped first).
@@ -340,21 +344,34 @@ def _map_phase(key: tuple) -> Snapshot:
     zf.setflags(write=False)
     areas = tuple(float(a) / 1e6 for a in areas_above(x, y, zf, levels))
     return Snapshot(job, _light(result), x, y, zf, levels, areas, None, {}, time.perf_counter() - t0,
-                    complete=False, cut_levels=tuple(edge_levels(zf, levels)))
+                    complete=False, cut_levels=tuple(edge_levels(zf, levels)), named_points=False)
 
 
 @pn.cache(max_items=CACHE_SIZE, policy="LRU")
 def _point_phase(key: tuple) -> tuple:
-    """The histories of ``Job(*key)`` at the named points and the selected observer, without the grid:
-    (light result, selected observer, approach-reference-point spectra, seconds)."""
+    """The histories of ``Job(*key)`` the panels show, without the grid: at the approach reference point
+    (every component, its EPNL) and at the selected observer. (light points, EPNL by component, selected
+    observer, approach-reference-point spectra, seconds)."""
     job = Job(*key)
     t0 = time.perf_counter()
     _check_job(job)
-    result = msc.evaluate(replace(job.scenario(), grid=None))
-    obs = observer_data(result, *job.observer)
-    arp = result.points.index("approach")
-    arp_spectra = {k: np.asarray(v[arp]) for k, v in result.points.spectrum_at_max.items()}
-    return _light(result), obs, arp_spectra, time.perf_counter() - t0
+    sc = replace(job.scenario(), grid=None, named_points=False)
+    pts = msc.point_histories(sc, Observers.approach_reference_point())
+    epnl = {k: float(v[0]) for k, v in pts.epnl.items()}
+    obs = observer_at(pts, sc, *job.observer)
+    arp_spectra = {k: np.asarray(v[0]) for k, v in pts.spectrum_at_max.items()}
+    return replace(pts, spl={}), epnl, obs, arp_spectra, time.perf_counter() - t0
+
+
+@pn.cache(max_items=CACHE_SIZE, policy="LRU")
+def _named_phase(key: tuple) -> tuple:
+    """The histories of ``Job(*key)`` (a :meth:`Job.point_key`) at every named point, as
+    ``model.scenario.evaluate`` computes them (the model's named-point stage): (light points, EPNL at
+    the approach reference point by component, seconds)."""
+    job = Job(*key)
+    t0 = time.perf_counter()
+    result = msc.evaluate(replace(job.scenario(), grid=None))  # the scenario checks its inputs
+    return replace(result.points, spl={}), dict(result.epnl), time.perf_counter() - t0
 
 
 @pn.cache(max_items=CACHE_SIZE, policy="LRU")
@@ -362,11 +379,21 @@ def _complete(key: tuple) -> Snapshot:
     job = Job(*key)
     _check_job(job)
     m = compute_map_snapshot(job)  # cached when the map phase ran first: the same grid metric array
-    pts, obs, arp_spectra, seconds = _point_phase(key)  # cached when it ran alongside the map phase
-    timing = {**m.result.timing_s, "points": pts.timing_s.get("points", seconds)}
-    result = replace(m.result, scenario=job.scenario(), points=pts.points, epnl=pts.epnl, timing_s=timing)
+    pts, epnl, obs, arp_spectra, seconds = _point_phase(key)  # cached when it ran alongside the map phase
+    timing = {**m.result.timing_s, "points": seconds}
+    result = replace(m.result, scenario=job.scenario(), points=pts, epnl=epnl, timing_s=timing)
     return replace(m, job=job, result=result, observer=obs, arp_spectra=arp_spectra,
-                   compute_s=m.compute_s + seconds, complete=True)
+                   compute_s=m.compute_s + seconds, complete=True, named_points=False)
+
+
+@pn.cache(max_items=CACHE_SIZE, policy="LRU")
+def _complete_named(key: tuple) -> Snapshot:
+    job = Job(*key)
+    snap = _complete(key)
+    pts, epnl, seconds = _named_phase(_key(job.point_key()))
+    timing = {**snap.result.timing_s, "named_points": seconds}
+    return replace(snap, result=replace(snap.result, points=pts, epnl=epnl, timing_s=timing),
+                   compute_s=snap.compute_s + seconds, named_points=True)
 
 
 def compute_map_snapshot(job: Job) -> Snapshot:
@@ -377,25 +404,38 @@ def compute_map_snapshot(job: Job) -> Snapshot:
     return snap if snap.job == job else replace(snap, job=job)
 
 
-def compute_points(job: Job) -> None:
+def compute_points(job: Job, named_points: bool = False) -> None:
     """The point phase of ``job`` into its cache (:func:`panel.cache`), without the map: run alongside the
-    map phase, so that :func:`compute_snapshot` then only joins the two. Raises InputError / model
-    exceptions."""
+    map phase, so that :func:`compute_view_snapshot` (with ``named_points``, :func:`compute_snapshot`) then
+    only joins the phases. Raises InputError / model exceptions."""
     _point_phase(_key(job))
+    if named_points:
+        _named_phase(_key(job.point_key()))
 
 
-def compute_snapshot(job: Job) -> Snapshot:
-    """Evaluate ``job`` completely (cached by the job, :func:`panel.cache`): the map phase (reused from
-    :func:`compute_map_snapshot`'s cache when present) and the histories at the named points and the
-    selected observer. Raises InputError / model exceptions."""
+def compute_view_snapshot(job: Job) -> Snapshot:
+    """What the panels show of ``job`` (cached by the job, :func:`panel.cache`): the map phase (reused
+    from :func:`compute_map_snapshot`'s cache when present), the histories at the approach reference point
+    (EPNL, spectra) and at the selected observer; ``named_points`` False (the airport's named points are
+    computed by :func:`compute_snapshot`, for the exports and the baseline comparison). Raises InputError
+    / model exceptions."""
     return _complete(_key(job))
 
 
+def compute_snapshot(job: Job) -> Snapshot:
+    """Evaluate ``job`` completely (cached by the job, :func:`panel.cache`): :func:`compute_view_snapshot`
+    with the histories at every named point (the approach reference point and the airport's named points,
+    ``model.scenario.evaluate``'s named-point stage). Raises InputError / model exceptions."""
+    return _complete_named(_key(job))
+
+
 def clear_cache() -> None:
-    """Forget the cached snapshots of both phases."""
+    """Forget the cached snapshots of every phase."""
     _map_phase.clear()
     _point_phase.clear()
+    _named_phase.clear()
     _complete.clear()
+    _complete_named.clear()
 
 
 #: Key of the warmed snapshot in ``pn.state.cache`` (Panel's cache shared by the sessions of a server).
@@ -547,7 +587,8 @@ class DashboardState(param.Parameterized):
 
     def __init__(self, compute=None, autostart=True, compute_map=None, **params):
         """``compute(job)`` returns the complete :class:`Snapshot`; ``compute_map(job)`` the map phase.
-        With neither given the two phases are :func:`compute_map_snapshot` then :func:`compute_snapshot`;
+        With neither given the two phases are :func:`compute_map_snapshot` then :func:`compute_view_snapshot`
+        (:func:`compute_snapshot` while a baseline is pinned);
         a ``compute`` without ``compute_map`` runs in one phase."""
         spacing = params.pop("grid_spacing", None)
         # the registries as they are now (a procedure or source registered after import is offered)
@@ -561,11 +602,10 @@ class DashboardState(param.Parameterized):
             self.grid_spacing = sp
             if not self.values:
                 self.values = PROCEDURES[self.procedure].defaults()
-        #: the point phase computed alongside the map phase once a preview has filled the model's caches of
-        #: the request (the default phases only)
-        self._prefetch_points = compute_points if compute is None and compute_map is None else None
+        #: the point phase computed alongside the preview and the map phase (the default phases only)
+        self._prefetch_points = self._default_points if compute is None and compute_map is None else None
         if compute is None:
-            compute = compute_snapshot
+            compute = self._default_compute
             compute_map = compute_map_snapshot if compute_map is None else compute_map
         self._compute = compute
         self._compute_map = compute_map
@@ -578,6 +618,15 @@ class DashboardState(param.Parameterized):
         self.param.watch(self._on_procedure, ["procedure"])
         if autostart:
             self.request()
+
+    def _default_compute(self, job: Job) -> Snapshot:
+        """The default point phase: what the panels show (:func:`compute_view_snapshot`), with the histories
+        at every named point while a baseline is pinned (:func:`compute_snapshot`: the comparison table
+        lists them)."""
+        return compute_snapshot(job) if self.baseline is not None else compute_view_snapshot(job)
+
+    def _default_points(self, job: Job) -> None:
+        compute_points(job, named_points=self.baseline is not None)
 
     # -- inputs ------------------------------------------------------------------------------------
     @property
@@ -653,14 +702,18 @@ class DashboardState(param.Parameterized):
         snap = self.snapshot
         if snap is None:
             return
-        if not getattr(snap, "complete", True):
+        named = self._prefetch_points is not None  # the default phases: a baseline has every named point
+        if not getattr(snap, "complete", True) or (named and not snap.named_points):
+            job = replace(snap.job, grid_spacing=float(self.grid_spacing)) if self.preview else snap.job
             try:  # a preview is pinned on the grid of the inputs
-                snap = self._compute(replace(snap.job, grid_spacing=float(self.grid_spacing)) if self.preview
-                                     else snap.job)
+                snap = compute_snapshot(job) if named else self._compute(job)
             except Exception as exc:  # noqa: BLE001 - shown to the user
                 self.error = f"cannot pin the baseline: {exc}"
                 return
         self.baseline = snap
+        shown = self.snapshot
+        if named and shown.complete and not shown.named_points and shown.job == snap.job:
+            self.snapshot = snap  # the design on screen, with its named points for the comparison table
 
     def clear_baseline(self) -> None:
         self.baseline = None
@@ -764,7 +817,7 @@ class DashboardState(param.Parameterized):
                         out = await first
                     else:
                         if phase == 2 and early is not None:
-                            await early  # then compute_snapshot joins the two cached phases
+                            await early  # then the point phase joins the cached phases
                         out = await asyncio.to_thread(self._safe, fn, job)
                     self._stamp(gen, STAMPS[phase][0])
                     await self._show(gen, job, out, phase)
@@ -800,7 +853,7 @@ class DashboardState(param.Parameterized):
     def _finish(self, gen: int, job: Job, out, phase: int = 2) -> None:
         """Show the result of ``phase`` (1 map, 2 complete) of request ``gen`` if it is the newest."""
         if gen != self.generation:
-            return  # an older request: cached by compute_snapshot, never shown
+            return  # an older request: cached, never shown
         if isinstance(out, BaseException):
             self._fail(gen, out, phase)
             return

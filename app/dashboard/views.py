@@ -488,15 +488,15 @@ class ExportsView(StateView):
                             "inputs" if rejected else "")
 
     def need(self):
-        """The complete snapshot of the inputs on screen (the point phase is computed here if the download is
-        asked for before it finished; it is cached)."""
+        """The complete snapshot of the inputs on screen with every named point (what the point phase has
+        not computed yet, e.g. the airport's named points, is computed here; it is cached)."""
         snap = self.state.snapshot
         if snap is None:
             raise RuntimeError("nothing computed yet")
         if self.state.rejected:
             raise RuntimeError("exports refused: the newest inputs were rejected (the plots show the last "
                                "valid inputs)")
-        if snap.complete:
+        if snap.complete and snap.named_points:
             return snap
         # a preview is exported on the grid of the inputs
         return compute_snapshot(replace(snap.job, grid_spacing=float(self.state.grid_spacing))

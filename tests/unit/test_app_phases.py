@@ -368,15 +368,14 @@ def test_point_histories_start_with_the_preview_at_a_lower_priority(monkeypatch)
         finally:
             log("map end", job)
 
-    def cpoints(job):
+    def cpoints(job, **kw):
         log("points start", job)
         if hasattr(os, "getpriority"):
             nice["points"] = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
-        return real_points(job)
+        return real_points(job, **kw)
 
     monkeypatch.setattr(state_mod, "compute_map_snapshot", cmap)
     monkeypatch.setattr(state_mod, "compute_points", cpoints)
-    job = Job(grid_spacing=SPACING, parameters=(("glide_slope", 3.35),))
 
     async def run():
         st = DashboardState(autostart=False, grid_spacing=SPACING, preview_spacing=PREVIEW)
@@ -395,6 +394,5 @@ def test_point_histories_start_with_the_preview_at_a_lower_priority(monkeypatch)
         assert nice["points"] >= os.getpriority(os.PRIO_PROCESS, 0) + state_mod.BACKGROUND_NICENESS or \
             nice["points"] == 19  # the niceness saturates at 19
     assert st.snapshot.complete and st.snapshot.job == st.job() and _glide(st.snapshot.job) == 3.35
-    ref = compute_snapshot(job)
-    assert st.snapshot.result.epnl == ref.result.epnl
-    assert np.array_equal(st.snapshot.z, ref.z)
+    ref = state_mod.compute_view_snapshot(st.job())  # no baseline pinned: the panels' point phase
+    assert st.snapshot is ref and not ref.named_points and ref.result.points.names == ("approach",)

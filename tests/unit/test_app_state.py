@@ -258,3 +258,46 @@ def test_release_memory_drops_the_cached_snapshots():
     S.release_memory()
     again = S.compute_map_snapshot(job)
     assert again.z is not first.z and np.array_equal(again.z, first.z)  # recomputed: the same map
+
+
+def test_panels_get_the_approach_point_and_exports_and_baselines_every_named_point():
+    """The point phase computes what the panels show: the histories at the approach reference point and
+    the selected observer. The airport's named points (listed by the metrics CSV, the report and the
+    comparison table) come with every export and, while a baseline is pinned, with every request; their
+    values are ``model.scenario.evaluate``'s."""
+    from app.dashboard.app import Dashboard
+    from app.dashboard.state import compute_view_snapshot
+    from model import scenario as msc
+    from model.geo import Observers
+
+    st = DashboardState(autostart=False, grid_spacing=SPACING)
+    dash = Dashboard(st)
+    st.set_value("glide_slope", 3.3)
+    snap = st.snapshot
+    assert snap.complete and not snap.named_points and snap.result.points.names == ("approach",)
+    full = compute_snapshot(snap.job)
+    assert full.named_points and full.z is snap.z and full.observer is snap.observer
+    names = Observers.named_points().names
+    assert set(names) < set(full.result.points.names)
+    ref = msc.evaluate(replace(snap.job.scenario(), grid=None))  # the CLI's named points
+    assert full.result.points.names == ref.points.names
+    assert np.array_equal(full.result.points.sel["total"], ref.points.sel["total"])
+    # the approach reference point alone gives the same EPNL; its SEL differs only by the emission
+    # samples the other observers add near them (refined path; < 1e-4 dB)
+    for k, v in ref.epnl.items():
+        assert snap.result.epnl[k] == v or (np.isnan(v) and np.isnan(snap.result.epnl[k]))
+    i = ref.points.index("approach")
+    assert abs(snap.result.points.sel["total"][0] - ref.points.sel["total"][i]) < 1e-4
+    # an export lists every named point although the panels' snapshot does not hold them
+    csv = dash.exports.csv_file("metrics")().getvalue()
+    assert all(f"SEL at {n}" in csv for n in names if n != "approach")
+    assert st.snapshot is snap  # the export did not change what is on screen
+    # pinned: the baseline and the design on screen carry every named point, and so does every request
+    st.pin_baseline()
+    assert st.baseline.named_points and st.snapshot.named_points
+    st.set_value("glide_slope", 3.1)
+    assert st.snapshot.named_points and "Märsta" in dash.baseline.compare.object
+    st.clear_baseline()
+    st.set_value("glide_slope", 3.2)
+    assert not st.snapshot.named_points
+    assert compute_view_snapshot(st.snapshot.job) is st.snapshot
