@@ -411,7 +411,7 @@ class DeltaMapFigure(_BaseMap):
     def update(self, snap, baseline_z) -> None:
         """Redraw the difference map (nothing to do when neither map nor baseline changed)."""
         if baseline_z is None or np.shape(baseline_z) != np.shape(snap.z):
-            if self._drawn != ("empty",):
+            if len(self._drawn) != 1:  # contours on screen (comparing the tuples would compare arrays)
                 X, Y = _mercator_grid(snap.x, snap.y)
                 self.contours.set(X, Y, np.full(np.shape(snap.z), np.nan), list(DELTA_BOUNDS), top=100.0,
                                   bottom=-100.0)

@@ -52,6 +52,11 @@ def test_louder_region_is_drawn_red(snap):
     r, _, b = _rgb(by_level[-6.0])  # the -6..-3 dB band (the quieter half)
     assert b > r + 40
     assert "red louder" in fig.note.text
+    # the baseline cleared: the difference map is emptied (it raised on comparing the drawn arrays)
+    fig.update(replace(snap, z=design), None)
+    assert all(len(np.ravel(np.concatenate([np.ravel(a) for a in x]) if len(x) else [])) == 0
+               for x in fig.contours.renderer.fill_renderer.data_source.data["xs"])
+    assert fig.note.text == "pin a baseline to compare"
 
 
 @pytest.fixture(scope="module")
