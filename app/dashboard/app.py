@@ -80,7 +80,7 @@ class Dashboard(pn.viewable.Viewer):
     started = param.Boolean(default=False, doc="The first computation was submitted")
 
     def __init__(self, state: DashboardState | None = None, **params):
-        if state is None:  # a served session: a coarse preview of the contours first
+        if state is None:  # a served session (a coarse preview first if $HUSHKIT_PREVIEW_SPACING asks)
             state = DashboardState(autostart=False, preview_spacing=default_preview_spacing())
         super().__init__(state=state, **params)
         st = self.state

@@ -20,10 +20,12 @@ tests, the ``hushkit report`` command). Rules (docs/DASHBOARD.md):
   point and the selected observer, EPNL; ``complete`` True; with a baseline pinned, :func:`compute_snapshot`
   adds every named point, which the comparison table lists). A newer request skips the point phase of an
   older one.
-* **preview**: with ``preview_spacing`` set (served sessions), the map phase on that coarser grid is
-  computed and shown first (``preview`` True, ``busy`` still True: never current); its stages are then
-  cached, and the point histories (:func:`compute_points`) are computed alongside the preview and the map
-  phase, in a second thread of lower priority; the map is still shown first.
+* **points alongside**: the point histories (:func:`compute_points`) are computed alongside the map
+  phase (and the preview), in a second thread of lower priority; when they are ready as the map phase
+  ends, the map and the points are shown together (one update of the page).
+* **preview**: with ``preview_spacing`` set (``$HUSHKIT_PREVIEW_SPACING``; off by default), the map
+  phase on that coarser grid is computed and shown first (``preview`` True, ``busy`` still True: never
+  current); its stages are then cached.
 
 A :class:`Snapshot` is everything the views draw: the model ``Result``, the gridded metric, contour areas,
 the selected observer's histories and the tables of :mod:`app.dashboard.tables`. ``DashboardState.timing``
@@ -117,18 +119,21 @@ OPTION_LABELS = {
 }
 
 
-#: Environment variable setting the grid spacing of the coarse preview map [m] (0: no preview).
+#: Environment variable setting the grid spacing of a coarse preview map [m] (unset or 0: no preview).
 PREVIEW_ENV = "HUSHKIT_PREVIEW_SPACING"
-#: Default grid spacing of the preview [m]: 9 times fewer observers than the default 200 m grid.
+#: A preview grid spacing [m] that suits the default 200 m grid (9 times fewer observers). Served sessions
+#: have no preview unless ``$HUSHKIT_PREVIEW_SPACING`` asks for one: on the 2-core machine the preview
+#: drew coarse contours 0.26 s sooner but delayed the full map and every other panel by 0.21 s (browser
+#: medians of 20 moves, docs/DASHBOARD.md).
 PREVIEW_SPACING = 600.0
 
 
 def default_preview_spacing() -> float | None:
-    """Preview grid spacing [m]: ``$HUSHKIT_PREVIEW_SPACING`` if set (0: None, no preview), else
-    :data:`PREVIEW_SPACING`."""
+    """Preview grid spacing [m] of served sessions: ``$HUSHKIT_PREVIEW_SPACING`` if set and not 0 (e.g.
+    :data:`PREVIEW_SPACING`), else None (no preview)."""
     raw = os.environ.get(PREVIEW_ENV, "").strip()
     if not raw:
-        return PREVIEW_SPACING
+        return None
     try:
         value = float(raw)
     except ValueError:
@@ -797,21 +802,23 @@ class DashboardState(param.Parameterized):
     async def _work(self, gen: int, job: Job, first: asyncio.Future) -> None:
         """The session's worker: the phases of a request (the first already running as ``first``), each
         shown in order, the rest of a request skipped once a newer one is pending; then the pending
-        request, if any (off the event loop). With a preview, the point histories are computed alongside
-        the preview and the map's grid, in a second thread that shares the request's trajectory, engine
+        request, if any (off the event loop). The point histories are computed alongside the preview and
+        the map's grid, in a second thread of lower priority that shares the request's trajectory, engine
         state and sources with them through the model's stage caches (a newer request does not stop that
-        thread: its result goes to the cache); otherwise the phases run one after the other."""
+        thread: its result goes to the cache). When they are ready as the map phase ends, the map and the
+        points are shown together."""
         try:
             while True:
                 phases = self._phases(job)
                 early = None  # the point phase, running alongside the preview and the map phase
-                if phases[0][0] == 0 and self._prefetch_points is not None:
+                if self._prefetch_points is not None and len(phases) > 1:
                     # the point histories need the trajectory, engine state and sources the preview
                     # computes first (the model's stage caches compute each once and make the other
                     # thread wait), not the grid's source sums and preparation: from then on they run on
                     # the second core, at a lower priority than the contours
                     early = asyncio.get_running_loop().run_in_executor(_POINTS_EXECUTOR, self._safe,
                                                                    self._prefetch_points, job)
+                held = None  # the map phase, held back to be shown with the point phase
                 for i, (phase, fn) in enumerate(phases):
                     if i == 0:
                         out = await first
@@ -820,6 +827,14 @@ class DashboardState(param.Parameterized):
                             await early  # then the point phase joins the cached phases
                         out = await asyncio.to_thread(self._safe, fn, job)
                     self._stamp(gen, STAMPS[phase][0])
+                    if (phase == 1 and early is not None and early.done() and self._pending is None
+                            and not isinstance(out, BaseException)):
+                        # the point histories are ready too: the map and the points reach the page in
+                        # one update (one layout and paint pass in the browser instead of two)
+                        held = out
+                        continue
+                    if held is not None and isinstance(out, BaseException):
+                        await self._show(gen, job, held, 1)  # the new map, then the point phase's error
                     await self._show(gen, job, out, phase)
                     if isinstance(out, BaseException) or self._pending is not None:
                         break  # an error, or a newer request wins
@@ -871,6 +886,8 @@ class DashboardState(param.Parameterized):
         else:
             self.param.update(snapshot=out, stale="", busy=False, preview=False, points_busy=False, **clear)
         self._times[STAMPS[phase][1]] = time.time()
+        if phase == 2:
+            self._times.setdefault("map_shown", self._times[STAMPS[phase][1]])  # shown together
         self._times["apply_ms"] = time.perf_counter() - t0  # [s] applying the result to every view
         self.timing = dict(self._times)
 

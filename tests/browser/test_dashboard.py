@@ -122,7 +122,7 @@ def test_slider_changes_contours_and_metrics(tab, artifacts):
         server = _server_times(tab)
         rel = {k: round(v - t0, 1) for k, v in server.items() if isinstance(v, float) and k != "apply_ms"}
         moves.append({"cached": i >= (n_new or 4), "points_state_when_contours_drawn": points_then,
-                      "epnl_when_contours_drawn": epnl_then,
+                      "epnl_when_contours_drawn": epnl_then, "epnl_before": epnl0,
                       "contours_patched_ms": round(hk["patch"][0] - t0, 1) if hk["patch"] else None,
                       "contours_painted_ms": round(hk["paint"][0] - t0, 1) if hk["paint"] else None,
                       # with a preview, the first drawing is the coarse grid's and the last the full grid's
@@ -134,12 +134,16 @@ def test_slider_changes_contours_and_metrics(tab, artifacts):
         assert hk["patch"], "the contour data was not patched in the browser"
         assert _map_md5(tab) != png0, "the contour map did not redraw"
     tab.shot("browser_slider.png")
-    # two phases in the browser: with the new contours on screen the point panels were still computing
-    # (and their metrics not shown as numbers) in at least one new-input move; never "current" with an
-    # old EPNL while the histories were computing
-    pending = [m for m in moves if not m["cached"] and m["points_state_when_contours_drawn"] != "current"]
-    assert pending, "the map phase was never shown before the point phase"
-    assert all("…" in m["epnl_when_contours_drawn"] for m in pending)
+    # the new contours are drawn either with the point panels still computing (their metrics not shown
+    # as numbers) or together with them (map and points in one update): never with the previous EPNL
+    # labelled current
+    for m in moves:
+        if m["cached"]:
+            continue
+        if m["points_state_when_contours_drawn"] != "current":
+            assert "…" in m["epnl_when_contours_drawn"], m
+        elif slider == "glide_slope":  # 0.1 deg moves the EPNL at the approach reference point
+            assert m["epnl_when_contours_drawn"] != m["epnl_before"], m
 
     def med(key, cached):
         v = [m[key] for m in moves if m["cached"] == cached and m[key] is not None]

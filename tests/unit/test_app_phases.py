@@ -396,3 +396,91 @@ def test_point_histories_start_with_the_preview_at_a_lower_priority(monkeypatch)
     assert st.snapshot.complete and st.snapshot.job == st.job() and _glide(st.snapshot.job) == 3.35
     ref = state_mod.compute_view_snapshot(st.job())  # no baseline pinned: the panels' point phase
     assert st.snapshot is ref and not ref.named_points and ref.result.points.names == ("approach",)
+
+
+def _run_default(monkeypatch, cmap=None, cview=None, value=3.45):
+    """One served-style request through the default phases (no preview), with the map and point functions
+    optionally wrapped; returns (state, [(complete, busy, points_busy) of every snapshot shown])."""
+    import app.dashboard.state as state_mod
+
+    if cmap is not None:
+        monkeypatch.setattr(state_mod, "compute_map_snapshot", cmap(state_mod.compute_map_snapshot))
+    if cview is not None:
+        monkeypatch.setattr(state_mod, "compute_view_snapshot", cview(state_mod.compute_view_snapshot))
+
+    async def run():
+        st = DashboardState(autostart=False, grid_spacing=SPACING)
+        seen = []
+        st.param.watch(lambda e: seen.append((e.new.complete, st.busy, st.points_busy)), "snapshot")
+        st.set_value("glide_slope", value)
+        t0 = time.perf_counter()
+        while (st.busy or st.points_busy) and time.perf_counter() - t0 < 60:
+            await asyncio.sleep(0.02)
+        return st, seen
+
+    return _run_async(run)
+
+
+def test_map_and_points_ready_together_are_shown_in_one_update(monkeypatch):
+    """The point histories run alongside the map phase; when they are ready as the map phase ends, the
+    page gets one update with both (the map is never shown alone then)."""
+    import app.dashboard.state as state_mod
+
+    done = threading.Event()
+    real_points = state_mod.compute_points
+
+    def cpoints(job, **kw):
+        try:
+            return real_points(job, **kw)
+        finally:
+            done.set()
+
+    monkeypatch.setattr(state_mod, "compute_points", cpoints)
+
+    def cmap(real_map):
+        def f(job):
+            out = real_map(job)
+            assert done.wait(30.0)  # the points finish first
+            time.sleep(0.05)  # ... and their thread has returned
+            return out
+        return f
+
+    st, seen = _run_default(monkeypatch, cmap=cmap)
+    assert seen == [(True, False, False)]  # one update: map and points, current
+    assert st.snapshot.complete and _glide(st.snapshot.job) == 3.45 and st.error == ""
+    assert st.timing["map_shown"] == st.timing["points_shown"]
+
+
+def test_points_failing_after_a_held_map_still_show_the_new_map(monkeypatch):
+    """If the point phase fails after the map was held back for it, the new map is shown and the point
+    panels say the histories are not available (the map phase's own result is never lost)."""
+    import app.dashboard.state as state_mod
+
+    def cview(real_view):
+        def f(job):
+            raise RuntimeError("point phase failed")
+        return f
+
+    done = threading.Event()
+    real_points = state_mod.compute_points
+
+    def cpoints(job, **kw):
+        try:
+            return real_points(job, **kw)
+        finally:
+            done.set()
+
+    monkeypatch.setattr(state_mod, "compute_points", cpoints)
+
+    def cmap(real_map):
+        def f(job):
+            out = real_map(job)
+            assert done.wait(30.0)
+            time.sleep(0.05)
+            return out
+        return f
+
+    st, seen = _run_default(monkeypatch, cmap=cmap, cview=cview, value=3.15)
+    assert seen and seen[-1][0] is False  # the map phase, shown
+    assert _glide(st.snapshot.job) == 3.15 and not st.snapshot.complete
+    assert "point phase failed" in st.error and not st.busy and not st.points_busy
