@@ -1,6 +1,8 @@
 #!/usr/bin/env python
 """Dashboard costs without a browser, split the way a slider move is: the model's map phase and point
-phase (``model.scenario.evaluate`` without / with the named points), the dashboard's own work around
+phase (``model.scenario.evaluate`` without / with the named points), the dashboard's phases (the map
+phase; the point phase the panels show, at the approach reference point and the selected observer; the
+airport's named points the exports and the baseline comparison add), the dashboard's own work around
 them (grid metric and areas, applying each phase to the figures of a document), the change message the
 server sends (events, JSON and binary bytes, serialisation time), a cached request round trip and the
 static report.
@@ -45,6 +47,7 @@ def main() -> None:
         clear_cache,
         compute_map_snapshot,
         compute_snapshot,
+        compute_view_snapshot,
         default_grid_spacing,
     )
     from app.report import report_html
@@ -61,7 +64,7 @@ def main() -> None:
     base = Job(grid_spacing=spacing)
     compute_snapshot(base)  # warm-up: engine deck, absorption tables, first trajectory
     slopes = (3.1, 3.2, 3.3)  # the model alone
-    model_map, model_points, map_snap, full_snap = [], [], [], []
+    model_map, model_points, map_snap, full_snap, named_snap = [], [], [], [], []
     for g in slopes:
         job = replace(base, parameters=(("glide_slope", g),))
         sc = job.scenario()
@@ -73,12 +76,15 @@ def main() -> None:
         job = replace(base, parameters=(("glide_slope", g),))
         t, _ = _timed(lambda job=job: compute_map_snapshot(job))
         map_snap.append(t)
-        t, _ = _timed(lambda job=job: compute_snapshot(job))
+        t, _ = _timed(lambda job=job: compute_view_snapshot(job))  # what the panels show
         full_snap.append(t)
+        t, _ = _timed(lambda job=job: compute_snapshot(job))  # + every named point (exports, baseline)
+        named_snap.append(t)
     res["model_map_phase_ms"] = statistics.median(model_map)
     res["model_point_phase_ms"] = statistics.median(model_points)
     res["map_phase_ms"] = statistics.median(map_snap)
     res["point_phase_ms"] = statistics.median(full_snap)
+    res["named_points_ms"] = statistics.median(named_snap)
     # the dashboard's own part of the map phase (grid metric, contour areas): the model cached
     job = replace(base, parameters=(("glide_slope", 2.9),))
     res["map_phase_dashboard_only_ms"] = median_ms(lambda: (clear_cache(), compute_map_snapshot(job)), repeat=7)
@@ -92,7 +98,7 @@ def main() -> None:
     events: list = []
     doc.on_change(events.append)
     jobs = [replace(base, parameters=(("glide_slope", g),)) for g in (2.9, 2.8)]
-    phases = [(compute_map_snapshot(j), compute_snapshot(j)) for j in jobs]
+    phases = [(compute_map_snapshot(j), compute_view_snapshot(j)) for j in jobs]
     apply1, apply2, msg1, msg2 = [], [], [], []
 
     def message(evts):
@@ -133,7 +139,7 @@ def main() -> None:
         st2.values = {**st2.values, "glide_slope": 2.9 if st2.values["glide_slope"] == 2.8 else 2.8}
 
     res["cached_request_round_trip_ms"] = median_ms(cached_request, repeat=7, warmup=1)
-    a, b = phases[0][1], phases[1][1]
+    a, b = compute_snapshot(jobs[0]), compute_snapshot(jobs[1])  # the report lists every named point
     res["report_html_ms"] = median_ms(lambda: report_html(a, b), repeat=3, warmup=0)
     print(json.dumps({k: (round(v, 2) if isinstance(v, float) else
                           {kk: round(vv, 2) if isinstance(vv, float) else vv for kk, vv in v.items()}

@@ -884,6 +884,9 @@ class DashboardState(param.Parameterized):
             self.param.update(snapshot=out, stale="", busy=False, preview=False,
                               points_busy=not getattr(out, "complete", True), **clear)
         else:
+            if "model_map_phase" not in self._times:  # the map phase was shown with the points
+                model = getattr(getattr(out, "result", None), "timing_s", None) or {}
+                self._times["model_map_phase"] = {k: float(v) for k, v in model.items() if k != "points"}
             self.param.update(snapshot=out, stale="", busy=False, preview=False, points_busy=False, **clear)
         self._times[STAMPS[phase][1]] = time.time()
         if phase == 2:
