@@ -520,13 +520,15 @@ def grid_exposure_kernel(chain, source: SourceSpectrum | None, positions, height
     Raises
     ------
     ValueError
-        Parts on different grids, a flight-frame part with a phi axis the broadband part lacks, or blocks
-        not covering every observer once.
+        No part at all, parts on different grids, a flight-frame part with a phi axis the broadband part
+        lacks, or blocks not covering every observer once.
 
     References
     ----------
     [Thoma2022] §3.2; [IEC61672-1] (A-weighting); [ISO1996-1] (sound exposure).
     """
+    if source is None and tones is None and flight is None:
+        raise ValueError("nothing to propagate: give a broadband, tonal or flight-frame part")
     if tonal:
         source, tones = None, source if tones is None else _sum(source, tones)
     if source is None and tones is None:

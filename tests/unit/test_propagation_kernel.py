@@ -118,3 +118,13 @@ def test_unsupported_cases_are_named():
     hills = pos.copy()
     hills[0, 2] = 30.0
     assert "altitudes" in kernel.unsupported_reason(chain, src, hills, h)
+
+
+def test_no_part_to_propagate_is_a_clear_error():
+    """Called without a broadband, tonal or flight-frame part the kernel says so (it raised an
+    AttributeError on the missing part before)."""
+    obs = np.array([[1000.0, 0.0, 1.2]])
+    with pytest.raises(ValueError, match="nothing to propagate"):
+        kernel.grid_exposure_kernel(None, None, obs, np.array([1.2]))
+    with pytest.raises(ValueError, match="nothing to propagate"):
+        kernel.grid_exposure_kernel(None, None, obs, np.array([1.2]), tone_phi_factor=np.ones(PHI_GRID.size))
