@@ -118,7 +118,7 @@ def flight_path_angle(vertical_speed, tas):
     return np.arcsin(np.clip(np.asarray(vertical_speed, float) / np.asarray(tas, float), -1.0, 1.0))
 
 
-def infer_configuration(cas, aircraft: Aircraft, vfe=None, margin: float = 20 * KT, descending=True):
+def infer_configuration(cas, aircraft: Aircraft, vfe=None, margin: float = 20 * KT):
     """Configuration index per sample when the recording has none.
 
     The most extended approach configuration (0, 1, 2, 3, FULL) whose placard speed VFE exceeds CAS by at
@@ -136,8 +136,6 @@ def infer_configuration(cas, aircraft: Aircraft, vfe=None, margin: float = 20 * 
         (6 values, e.g. the A320's for an A320 recording).
     margin : float, optional
         Speed margin below VFE [m/s] (default 20 kt).
-    descending : bool, optional
-        Not used.
 
     Returns
     -------
