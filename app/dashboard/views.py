@@ -20,6 +20,7 @@ import html
 import io
 import json
 from dataclasses import replace
+from typing import ClassVar
 
 import numpy as np
 import panel as pn
@@ -275,7 +276,13 @@ class LazyView(StateView):
 
 # ---------------------------------------------------------------------------------------------- controls
 class ParameterSlider(pn.widgets.FloatSlider):
-    """The slider of one procedure parameter (a FloatSlider; the class names it in tests and CSS)."""
+    """The slider of one procedure parameter (a FloatSlider; the class names it in tests and CSS).
+
+    A new value is processed on the server's next tick: Panel otherwise waits 50 ms after a browser
+    change (``Syncable._debounce``) to gather more changes of the widget, which a slider sends in one
+    message anyway (``value`` and ``value_throttled`` together)."""
+
+    _priority_changes: ClassVar[list[str]] = ["value", "value_throttled"]
 
 
 def parameter_widget(p, value=None) -> ParameterSlider:

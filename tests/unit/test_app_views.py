@@ -65,3 +65,28 @@ def test_the_warmed_snapshot_is_shown_with_the_first_page():
         pn.state.cache.pop(WARM_KEY, None)
     assert calls == [] and st.snapshot is warm and not st.busy
     assert "color:#1a7f37'>current" in d.status.html.object
+
+
+def test_a_parameter_slider_change_is_processed_on_the_next_tick(monkeypatch):
+    """A procedure slider's new value from the browser is handled on the server's next tick, not after
+    Panel's 50 ms gathering delay (``Syncable._debounce``) that other widgets keep (measured: the request
+    started 60 ms after the key press, 15-30 ms without the delay)."""
+    import panel as pn
+    from bokeh.document import Document
+
+    from app.dashboard.views import ParameterSlider
+
+    def scheduled(widget) -> list:
+        doc = Document()
+        model = widget.get_root(doc)
+        doc.add_root(model)
+        calls = []
+        monkeypatch.setattr(Document, "session_context", property(lambda self: object()), raising=False)
+        monkeypatch.setattr(doc, "add_timeout_callback", lambda cb, ms: calls.append(("after", ms)))
+        monkeypatch.setattr(pn.state, "execute", lambda cb, schedule=False: calls.append(("next tick", schedule)))
+        widget._server_change(doc, model.ref["id"], None, "value_throttled", 0.5, 0.6)
+        monkeypatch.undo()
+        return calls
+
+    assert scheduled(ParameterSlider(start=0.0, end=1.0, value=0.5)) == [("next tick", True)]
+    assert scheduled(pn.widgets.FloatSlider(start=0.0, end=1.0, value=0.5)) == [("after", 50)]  # Panel's default
