@@ -498,7 +498,6 @@ def _check_job(job: Job) -> tuple:
 
 
 
-#: Time stamps of each phase: (computed, shown).
 #: Niceness added to the threads computing the point histories alongside the preview and the map (Linux
 #: schedules threads one by one): on the 2 shared cores the contours, which the user waits for first,
 #: take precedence over the histories when both want the same core.
@@ -521,6 +520,7 @@ _POINTS_EXECUTOR = ThreadPoolExecutor(max_workers=2, thread_name_prefix="hushkit
                                       initializer=_background_priority)
 
 
+#: Time stamps of each phase: (computed, shown).
 STAMPS = {0: ("preview_done", "preview_shown"), 1: ("map_done", "map_shown"), 2: ("points_done", "points_shown")}
 
 
@@ -812,7 +812,7 @@ class DashboardState(param.Parameterized):
                 phases = self._phases(job)
                 early = None  # the point phase, running alongside the preview and the map phase
                 if self._prefetch_points is not None and len(phases) > 1:
-                    # the point histories need the trajectory, engine state and sources the preview
+                    # the point histories need the trajectory, engine state and sources the first phase
                     # computes first (the model's stage caches compute each once and make the other
                     # thread wait), not the grid's source sums and preparation: from then on they run on
                     # the second core, at a lower priority than the contours
