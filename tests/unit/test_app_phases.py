@@ -398,15 +398,32 @@ def test_point_histories_start_with_the_preview_at_a_lower_priority(monkeypatch)
     assert st.snapshot is ref and not ref.named_points and ref.result.points.names == ("approach",)
 
 
-def _run_default(monkeypatch, cmap=None, cview=None, value=3.45):
-    """One served-style request through the default phases (no preview), with the map and point functions
-    optionally wrapped; returns (state, [(complete, busy, points_busy) of every snapshot shown])."""
+def _run_default(monkeypatch, cview=None, value=3.45):
+    """One served-style request through the default phases (no preview) in which the map phase ends only
+    after the point histories running alongside it have finished (the case where both are shown
+    together), with the panels' point phase optionally replaced; returns (state, [(complete, busy,
+    points_busy) of every snapshot shown])."""
     import app.dashboard.state as state_mod
 
-    if cmap is not None:
-        monkeypatch.setattr(state_mod, "compute_map_snapshot", cmap(state_mod.compute_map_snapshot))
+    done = threading.Event()
+    real_points, real_map = state_mod.compute_points, state_mod.compute_map_snapshot
+
+    def cpoints(job, **kw):
+        try:
+            return real_points(job, **kw)
+        finally:
+            done.set()
+
+    def cmap(job):
+        out = real_map(job)
+        assert done.wait(30.0)  # the points finish first
+        time.sleep(0.05)  # ... and their thread has returned
+        return out
+
+    monkeypatch.setattr(state_mod, "compute_points", cpoints)
+    monkeypatch.setattr(state_mod, "compute_map_snapshot", cmap)
     if cview is not None:
-        monkeypatch.setattr(state_mod, "compute_view_snapshot", cview(state_mod.compute_view_snapshot))
+        monkeypatch.setattr(state_mod, "compute_view_snapshot", cview)
 
     async def run():
         st = DashboardState(autostart=False, grid_spacing=SPACING)
@@ -424,28 +441,7 @@ def _run_default(monkeypatch, cmap=None, cview=None, value=3.45):
 def test_map_and_points_ready_together_are_shown_in_one_update(monkeypatch):
     """The point histories run alongside the map phase; when they are ready as the map phase ends, the
     page gets one update with both (the map is never shown alone then)."""
-    import app.dashboard.state as state_mod
-
-    done = threading.Event()
-    real_points = state_mod.compute_points
-
-    def cpoints(job, **kw):
-        try:
-            return real_points(job, **kw)
-        finally:
-            done.set()
-
-    monkeypatch.setattr(state_mod, "compute_points", cpoints)
-
-    def cmap(real_map):
-        def f(job):
-            out = real_map(job)
-            assert done.wait(30.0)  # the points finish first
-            time.sleep(0.05)  # ... and their thread has returned
-            return out
-        return f
-
-    st, seen = _run_default(monkeypatch, cmap=cmap)
+    st, seen = _run_default(monkeypatch)
     assert seen == [(True, False, False)]  # one update: map and points, current
     assert st.snapshot.complete and _glide(st.snapshot.job) == 3.45 and st.error == ""
     assert st.timing["map_shown"] == st.timing["points_shown"]
@@ -454,33 +450,10 @@ def test_map_and_points_ready_together_are_shown_in_one_update(monkeypatch):
 def test_points_failing_after_a_held_map_still_show_the_new_map(monkeypatch):
     """If the point phase fails after the map was held back for it, the new map is shown and the point
     panels say the histories are not available (the map phase's own result is never lost)."""
-    import app.dashboard.state as state_mod
+    def failing(job):
+        raise RuntimeError("point phase failed")
 
-    def cview(real_view):
-        def f(job):
-            raise RuntimeError("point phase failed")
-        return f
-
-    done = threading.Event()
-    real_points = state_mod.compute_points
-
-    def cpoints(job, **kw):
-        try:
-            return real_points(job, **kw)
-        finally:
-            done.set()
-
-    monkeypatch.setattr(state_mod, "compute_points", cpoints)
-
-    def cmap(real_map):
-        def f(job):
-            out = real_map(job)
-            assert done.wait(30.0)
-            time.sleep(0.05)
-            return out
-        return f
-
-    st, seen = _run_default(monkeypatch, cmap=cmap, cview=cview, value=3.15)
+    st, seen = _run_default(monkeypatch, cview=failing, value=3.15)
     assert seen and seen[-1][0] is False  # the map phase, shown
     assert _glide(st.snapshot.job) == 3.15 and not st.snapshot.complete
     assert "point phase failed" in st.error and not st.busy and not st.points_busy
